@@ -22,6 +22,7 @@ from topsize.controllers.energy_management import ENERGY_MANAGEMENT
 from topsize.controllers.registry import CONTROLLERS
 from topsize.errors import TopsizeError
 from topsize.kernels import cycle as codegen
+from topsize.kernels.headroom import call_with_headroom
 from topsize.simulate.metrics import metrics_table, static_table
 from topsize.simulate.prepare import TopologyBatch, prepare_designs, prepare_topology
 from topsize.simulate.road import Common, CycleSteps, RoadTable, Totals
@@ -120,13 +121,15 @@ class Evaluator:
                 np.ascontiguousarray(batch.controller), status, totals, *finals.values(), record, trace_common,
                 trace_controller, *traces.values(), marks, snap_totals, *snaps.values())
         if mode == "rule":
-            (kernel.run_batch_full if record else kernel.run_batch_marked if marks.size else kernel.run_batch)(*args)
+            call_with_headroom(kernel.run_batch_full if record else kernel.run_batch_marked if marks.size
+                               else kernel.run_batch, *args)
         else:
             settings = self.components.controllers
             targets = np.full(n, np.nan) if targets is None else np.ascontiguousarray(targets, dtype=float)
-            kernel.run_batch_optimal(*args, codegen.DP if mode == "dp" else codegen.ECMS, not batch.topology.plug_in,
-                                     targets, settings.dp.commands if mode == "dp" else settings.ecms.commands,
-                                     settings.dp.levels, settings.ecms.factor_max, settings.ecms.iterations)
+            call_with_headroom(kernel.run_batch_optimal, *args, codegen.DP if mode == "dp" else codegen.ECMS,
+                               not batch.topology.plug_in, targets,
+                               settings.dp.commands if mode == "dp" else settings.ecms.commands,
+                               settings.dp.levels, settings.ecms.factor_max, settings.ecms.iterations)
         trace = None
         if record:
             trace = {"common": trace_common, "controller": trace_controller, **traces}
