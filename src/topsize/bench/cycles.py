@@ -96,8 +96,13 @@ def bench_command(
     workers: list[int] = typer.Option(None, "--workers", "-w", metavar="N", help="with --study: worker counts to time, once each "
                                       "(default: 1 and every usable core)"),
     scheduler: str = typer.Option(None, "--scheduler", metavar="ADDRESS", help="with --study: also time it on this Dask cluster"),
+    first_run: bool = typer.Option(False, "--first-run", help="instead: a fresh install's first `topsize optimise` "
+                                   "(built-in defaults, every cache empty, a child process; target 30 s)"),
 ) -> None:
-    """Measure simulation throughput (design-seconds simulated per second, one core), or a study's."""
+    """Measure simulation throughput (design-seconds simulated per second, one core), a study's, or a first run's."""
+    if first_run:
+        _bench_first_run(as_json)
+        return
     if study is not None:
         if scheduler is not None:
             from topsize.execution import check_scheduler_address
@@ -142,6 +147,25 @@ def bench_command(
         if performance:
             cells += [f"{r['cycle_us_per_design']:.1f}", f"{r['performance_us_per_design']:.1f}"]
         table.add_row(*cells)
+    output_console().print(table)
+
+
+def _bench_first_run(as_json: bool) -> None:
+    from topsize.bench.first_run import measure_first_run
+
+    StepProgress("bench --first-run").note("topsize optimise on the built-in defaults, every cache empty")
+    result = measure_first_run()
+    if as_json:
+        typer.echo(json.dumps({"results": [result]}))
+        return
+    table = Table(title="topsize bench --first-run: a fresh install's first optimise (built-in defaults, every cache "
+                        "empty)")
+    for column in ("command", "wall time (s)", "target (s)", "user CPU (s)", "system CPU (s)", "designs",
+                   "optimisation (s)"):
+        table.add_column(column, justify="right")
+    table.add_row(result["command"], f"{result['seconds']:.1f}", f"{result['target_seconds']:.0f}",
+                  f"{result['user_cpu_seconds']:.1f}", f"{result['system_cpu_seconds']:.1f}",
+                  f"{result['designs']:,}", f"{result['optimisation_seconds']:.1f}")
     output_console().print(table)
 
 
