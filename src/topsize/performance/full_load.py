@@ -29,6 +29,7 @@ import pandas as pd
 
 from topsize.components.base import pack
 from topsize.components.registry import COMPONENTS
+from topsize.kernels.headroom import call_with_headroom
 from topsize.kernels.performance import kernel_for
 from topsize.performance.settings import PerformanceSettings
 from topsize.performance.signals import PARAMS
@@ -135,9 +136,10 @@ class PerformanceEvaluator:
         kernel = kernel_for(batch.topology)
         mass = self.mass_kg(batch)
         out = np.zeros((batch.n, 1 + self.accel_from.size + self.grade_v.size))
-        kernel.figures_batch(self.speed, self.road_fixed, self.road_per_kg, mass, slip_coefficient(self.vehicle, mass),
-                             self.params(batch.topology), self.accel_from, self.accel_to, self.grade_v,
-                             self.grade_fixed, self.grade_rolling, *self._records(batch), out)
+        call_with_headroom(kernel.figures_batch, self.speed, self.road_fixed, self.road_per_kg, mass,
+                           slip_coefficient(self.vehicle, mass), self.params(batch.topology), self.accel_from,
+                           self.accel_to, self.grade_v, self.grade_fixed, self.grade_rolling, *self._records(batch),
+                           out)
         return out
 
     def table(self, batch) -> pd.DataFrame:
@@ -162,8 +164,9 @@ class PerformanceEvaluator:
         kernel = kernel_for(batch.topology)
         mass = self.mass_kg(batch)
         out = np.zeros((batch.n, self.speed.size, len(CURVE_FIELDS)))
-        kernel.curves_batch(self.speed, self.road_fixed, self.road_per_kg, mass, slip_coefficient(self.vehicle, mass),
-                            self.params(batch.topology), *self._records(batch), out)
+        call_with_headroom(kernel.curves_batch, self.speed, self.road_fixed, self.road_per_kg, mass,
+                           slip_coefficient(self.vehicle, mass), self.params(batch.topology), *self._records(batch),
+                           out)
         curves = {name: out[:, :, j] for j, name in enumerate(CURVE_FIELDS)}
         curves["speed_mps"] = self.speed
         curves["road_n"] = self.road_fixed[None, :] + mass[:, None] * self.road_per_kg[None, :]
