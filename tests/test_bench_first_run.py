@@ -60,3 +60,14 @@ def test_the_command_is_the_console_script_beside_the_interpreter_when_there_is_
         assert command[0] == str(script)
     else:
         assert command[:3] == [sys.executable, "-m", "topsize"]
+
+
+@pytest.mark.parametrize("extra", [["--study", "thesis-ch5"], ["--fronts"], ["-t", "ev"], ["--performance"],
+                                   ["--controller", "dp"], ["--workers", "2"]])
+def test_options_the_first_run_would_ignore_are_refused(extra, capsys):
+    from topsize.cli import main
+
+    assert main(["bench", "--first-run", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: bench --first-run:") and extra[0].lstrip("-") in err
+    assert err.count("\n") == 1

@@ -71,6 +71,7 @@ def test_the_evaluator_calls_its_kernel_through_the_headroom_frame(monkeypatch):
     monkeypatch.setattr(evaluate_module, "call_with_headroom", spy)
     vehicle = load_vehicle("thesis-e-segment")
     evaluator = Evaluator(vehicle, cycle_steps(vehicle, "nedc"), ComponentSet())
-    table = evaluator.evaluate([load_topology("cv")], np.zeros(1, dtype=np.int64), np.array([[50.0, 50.0, np.nan, np.nan]]))
+    sizes = np.array([[50.0, 50.0, np.nan, np.nan]])
+    table = evaluator.evaluate([load_topology("cv")], np.zeros(1, dtype=np.int64), sizes)
     assert calls == ["run_batch"]
     assert bool(table["feasible"].iloc[0])

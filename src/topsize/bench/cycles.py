@@ -101,6 +101,14 @@ def bench_command(
 ) -> None:
     """Measure simulation throughput (design-seconds simulated per second, one core), a study's, or a first run's."""
     if first_run:
+        given = {"--study": study is not None, "--fronts": fronts, "--topology": topology, "--case": case,
+                 "--workers": workers, "--scheduler": scheduler, "--performance": performance, "--quick": quick,
+                 "--controller": controller != "rule"}
+        ignored = [name for name, used in given.items() if used]
+        if ignored:
+            raise TopsizeError(f"bench --first-run: times the built-in `topsize optimise` as a new user's first run; "
+                               f"{', '.join(ignored)} would change nothing there: leave "
+                               f"{'it' if len(ignored) == 1 else 'them'} out (only --json goes with --first-run).")
         _bench_first_run(as_json)
         return
     if study is not None:
