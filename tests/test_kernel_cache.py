@@ -61,7 +61,7 @@ def test_an_unusable_cache_falls_back_to_a_temporary_one_with_one_warning(kind, 
     folder, err = _chosen(capsys)
     assert err.startswith("warning: ") and err.count("\n") == 1 and reason in err and "TOPSIZE_CACHE_DIR" in err
     assert folder in err and not folder.startswith(str(target)) and os.path.isdir(folder)
-    assert os.environ[cache.CACHE_ENV] == folder     # worker processes started later use it too
+    assert str(cache.configured_cache_dir()) == folder     # worker processes started later use it too
     if kind == "not a directory":
         assert target.read_text(encoding="utf-8") == "mine"
     else:

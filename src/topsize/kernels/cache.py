@@ -62,7 +62,8 @@ def cache_dir() -> Path:
     if fault is None:
         _CACHE.append(configured)
         return configured
-    fallback = Path(tempfile.mkdtemp(prefix="topsize-kernels-"))
+    base = Path(tempfile.mkdtemp(prefix="topsize-kernels-"))
+    fallback = base / "kernels"   # what configured_cache_dir() gives a worker process started with base
     second = unusable(fallback)
     if second is not None:
         raise TopsizeError(f"the kernel cache {configured} cannot be used ({fault}), nor a temporary folder "
@@ -71,8 +72,8 @@ def cache_dir() -> Path:
     print(f"warning: the kernel cache {configured} cannot be used ({fault}); compiling into the temporary "
           f"folder {fallback} for this run (kernels are compiled again next time). Set {CACHE_ENV} to a "
           f"writable folder to keep them.", file=sys.stderr)
-    os.environ[CACHE_ENV] = str(fallback)
-    atexit.register(shutil.rmtree, fallback, ignore_errors=True)
+    os.environ[CACHE_ENV] = str(base)
+    atexit.register(shutil.rmtree, base, ignore_errors=True)
     _CACHE.append(fallback)
     return fallback
 

@@ -16,6 +16,7 @@ from topsize.config import OptimiseConfig, config_from_mapping, load_optimise_co
 from topsize.errors import TopsizeError
 from topsize.execution import check_scheduler_option, open_executor, plan_workers, usable_cores
 from topsize.execution.batches import MIN_CHUNK_WORK, SplitBatches
+from topsize.kernels.warm import warm_kernels
 from topsize.sizing.problem import JournalledProblem
 from topsize.sizing.design import Design
 from topsize.sizing.run import Outcome, build_problem, check_config, front_record, run_optimisation, seed_spread
@@ -88,6 +89,7 @@ def with_front_check(config: OptimiseConfig, check_front: bool, stride: int | No
 def _optimise(cfg: OptimiseConfig, problem, workers: int | None, scheduler: str | None) -> Outcome:
     """Run the optimisation with its large batches split over workers (:class:`SplitBatches`)."""
     core = problem.problem if isinstance(problem, JournalledProblem) else problem
+    warm_kernels(core.evaluator, core.topologies, workers or usable_cores())
     core.splitter = SplitBatches(lambda: _executor(workers, scheduler))
     try:
         outcome = run_optimisation(cfg, problem=problem)
