@@ -40,7 +40,8 @@ def optimise_command(
                                      "config's check_front, else 5)"),
     technology: str = typer.Option(None, "--technology", help="technology set: thesis-2014, 2022 or a file (default: the config's)"),
     workers: int = typer.Option(None, "--workers", "-w", metavar="N", help="local worker processes for large batches "
-                                "(default: every usable core, started only when a batch is large enough; 1: this process)",
+                                "and for compiling a first run's kernels (default: every usable core, started only when "
+                                "a batch is large enough or kernels are missing; 1: this process)",
                                 show_default=False),
     scheduler: str = typer.Option(None, "--scheduler", metavar="ADDRESS", help="simulate large batches on the Dask "
                                   "cluster whose scheduler is at this address, e.g. tcp://HOST:8786"),
@@ -89,7 +90,7 @@ def with_front_check(config: OptimiseConfig, check_front: bool, stride: int | No
 def _optimise(cfg: OptimiseConfig, problem, workers: int | None, scheduler: str | None) -> Outcome:
     """Run the optimisation with its large batches split over workers (:class:`SplitBatches`)."""
     core = problem.problem if isinstance(problem, JournalledProblem) else problem
-    warm_kernels(core.evaluator, core.topologies, workers or usable_cores())
+    warm_kernels(core.evaluator, core.topologies, min(workers or usable_cores(), usable_cores()))
     core.splitter = SplitBatches(lambda: _executor(workers, scheduler))
     try:
         outcome = run_optimisation(cfg, problem=problem)
