@@ -215,10 +215,11 @@ def _outer_loop(arrangement: Arrangement, controller_state: type) -> str:
         loops.append(_rule_loop(args, arrangement, suffix, step_end, design_end, marked))
     return f'''
 # ---- generated outer loops: the rule-based controller ----
-# the junction's compiled respond, called once per step. Calling inlined(respond.py_func) instead makes the
-# rule-based kernels 1.4-2.1 times faster (cv, ev, the P2, power-split and two-motor hybrids) with the same bits,
-# but numba's IR inlining deep-copies the junction's whole call tree: a fresh install's first `topsize optimise`
-# took 81 s instead of 43 s with every cache empty, against the 30 s a first run may take
+# the junction's respond inlined into the loop over steps (1.3-2.1 times faster rule-based kernels than a call per
+# step, the same bits); its compile cost on a first run, with the headroom frame and the kernels compiled side by
+# side (topsize.kernels.headroom, .warm): 19.7-22.2 s against 16.4-20.9 s for the default optimise, every cache
+# empty. The optimal loop, which tries several commands per step, keeps calling the compiled respond.
+respond_inline = inlined(respond.py_func)
 {"".join(loops)}'''
 
 
@@ -243,7 +244,7 @@ def _design{suffix}(i, {args}):
         road = road_at(t, speed, accel, force_fixed, force_per_kg, base_gear, veh, mass_kg[i])
         pre = demand(r, s, road)
         sc, cmd = CONTROLLER.command(rc, sc, observe(r, s, road, pre))
-        s, f, common, fail = respond(r, s, road, pre, cmd)
+        s, f, common, fail = respond_inline(r, s, road, pre, cmd)
 {step_end}
 {design_end}
 '''
