@@ -14,6 +14,8 @@ proportional correction alone leaves as a steady discharge.
 
 from __future__ import annotations
 
+import numpy as np
+
 from topsize.components.base import inlined
 
 
@@ -32,6 +34,8 @@ def correction_terms(settings, ctx, prepared: dict, battery: str) -> dict:
     ``battery`` (its size in kWh)."""
     battery_j = prepared[battery].size * 3.6e6
     mass_kg = ctx.vehicle.glider_kg + ctx.vehicle.payload_kg + sum(p.mass_kg for p in prepared.values())
+    with np.errstate(divide="ignore"):   # a design without a battery is invalid: its infinite term is never read
+        soc_per_v2 = settings.kinetic_share * 0.5 * mass_kg / battery_j
     return dict(soc_target=settings.soc_target, soc_low=settings.soc_low, soc_high=settings.soc_high,
                 charge_w_per_soc=battery_j / settings.charge_time_s, integral_time_s=settings.integral_time_s,
-                soc_per_v2=settings.kinetic_share * 0.5 * mass_kg / battery_j)
+                soc_per_v2=soc_per_v2)
