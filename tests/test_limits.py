@@ -29,7 +29,9 @@ def _peak_bytes(call) -> int:
 
 @pytest.fixture(scope="module", autouse=True)
 def _compiled():
-    simulate("thesis-e-segment", "nedc", [EV])  # compile (or load) the kernel outside the measurements
+    # compile (or load) the kernels outside the measurements: the EV's lean loop and the PHEV's trace loop
+    simulate("thesis-e-segment", "nedc", [EV])
+    trace("thesis-e-segment", "nedc", PHEV)
 
 
 @pytest.mark.parametrize(("designs", "repeat", "traced"), [(1, 200, False), (1, 200, True),
