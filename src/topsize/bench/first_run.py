@@ -49,7 +49,7 @@ def measure_first_run() -> dict:
         raise TopsizeError(f"bench --first-run: `{' '.join(command)}` ended with exit code {done.returncode}: "
                            f"{done.stderr.strip()[-600:]}")
     answer = json.loads(done.stdout)
-    return {"command": " ".join(Path(command[0]).name if i == 0 else part for i, part in enumerate(command)),
+    return {"command": " ".join([Path(command[0]).name, *command[1:]]),
             "seconds": wall, "target_seconds": TARGET_SECONDS,
             "user_cpu_seconds": after.ru_utime - before.ru_utime,
             "system_cpu_seconds": after.ru_stime - before.ru_stime,
