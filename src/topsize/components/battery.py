@@ -59,7 +59,8 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from topsize.components.base import ComponentSpec, Production, Prepared, Size, inlined, pack, record_dtype, signals
+from topsize.components.base import (ComponentSpec, Production, Prepared, Size, compiled, inlined, pack, record_dtype,
+                                     signals)
 from topsize.components.part_catalogue import module_counts
 from topsize.components.scale import SizeBounds
 
@@ -216,11 +217,9 @@ def open_circuit_voltage(soc, table):
 
 @inlined
 def current_for_power(p_terminal_w, u_ocv, r_ohm):
-    """Rint current for a terminal power (positive discharging); NaN when beyond the maximum power."""
-    disc = u_ocv * u_ocv - 4.0 * r_ohm * p_terminal_w
-    if disc < 0.0:
-        return np.nan
-    return (u_ocv - np.sqrt(disc)) / (2.0 * r_ohm)
+    """Rint current for a terminal power (positive discharging); NaN when beyond the maximum power (the square
+    root of a negative discriminant is NaN under NumPy's error model: no branch, so that a loop of it vectorises)."""
+    return (u_ocv - np.sqrt(u_ocv * u_ocv - 4.0 * r_ohm * p_terminal_w)) / (2.0 * r_ohm)
 
 
 @inlined
@@ -265,14 +264,20 @@ def limits(r, s):
     """Terminal power at the charge and discharge current limits (W, charging negative); a full
     battery takes no charge."""
     u = open_circuit_voltage(s.soc, r.ocv_v)
-    i_chg = min(r.i_chg_a, max((1.0 - s.soc) * r.q_as, 0.0))
+    i_chg = charge_current_limit_a(r, s.soc)
     return terminal_power_w(-i_chg, u, r.r_ohm), terminal_power_w(r.i_dis_a, u, r.r_ohm)
+
+
+@inlined
+def charge_current_limit_a(r, soc):
+    """The charge current the pack takes at ``soc`` (A): its limit, and no more than fills it within the step."""
+    return min(r.i_chg_a, max((1.0 - soc) * r.q_as, 0.0))
 
 
 @inlined
 def current_limits(r, s):
     """(-charge current limit, discharge current limit) in A."""
-    return -min(r.i_chg_a, max((1.0 - s.soc) * r.q_as, 0.0)), r.i_dis_a
+    return -charge_current_limit_a(r, s.soc), r.i_dis_a
 
 
 @inlined
@@ -320,14 +325,42 @@ def transit(r, level, p_terminal_w):
 
     A charge beyond the charge limit is held at it (the junction brakes the rest by friction, or the source
     gives less); a discharge beyond the discharge limit, or below the SOC window, is infeasible."""
-    u = open_circuit_voltage(level, r.ocv_v)
-    i = current_for_power(p_terminal_w, u, r.r_ohm)
-    i_chg = min(r.i_chg_a, max((1.0 - level) * r.q_as, 0.0))
-    if i < -i_chg:
-        i = -i_chg
-    after = level - i / r.q_as
-    ok = np.isfinite(i) and i <= r.i_dis_a * (1.0 + 1e-12) and r.soc_min <= after
+    return _transit_from(level, open_circuit_voltage(level, r.ocv_v), charge_current_limit_a(r, level), p_terminal_w,
+                         r.r_ohm, r.q_as, r.i_dis_a, r.soc_min)
+
+
+@inlined
+def _transit_from(level, u, i_chg, p_terminal_w, r_ohm, q_as, i_dis_a, soc_min):
+    """:func:`transit` from a level whose OCV ``u`` and charge-current limit ``i_chg`` are known, written without
+    branches (selects; ``i - i == 0`` is ``isfinite(i)``) so that a loop of it over a grid's levels vectorises."""
+    i = current_for_power(p_terminal_w, u, r_ohm)
+    i = -i_chg if i < -i_chg else i
+    after = level - i / q_as
+    ok = (i - i == 0.0) & (i <= i_dis_a * (1.0 + 1e-12)) & (soc_min <= after)
     return after, ok, u * i
+
+
+@inlined
+def transit_grid(r, lo, step, n_levels):
+    """What :func:`transit` computes from the level alone, at every level ``lo + j step`` of an energy
+    management's grid: (levels, OCV, charge-current limit)."""
+    levels, u, i_chg = np.empty(n_levels), np.empty(n_levels), np.empty(n_levels)
+    for j in range(n_levels):
+        levels[j] = lo + j * step
+        u[j] = open_circuit_voltage(levels[j], r.ocv_v)
+        i_chg[j] = charge_current_limit_a(r, levels[j])
+    return levels, u, i_chg
+
+
+@compiled
+def transit_levels(r, grid, p_terminal_w, after):
+    """Into ``after``: :func:`transit`'s charge from every level of ``grid`` at ``p_terminal_w``, NaN where it
+    is infeasible (the same bits as :func:`transit`, one vectorised loop)."""
+    levels, u, i_chg = grid
+    r_ohm, q_as, i_dis_a, soc_min = r.r_ohm, r.q_as, r.i_dis_a, r.soc_min
+    for j in range(levels.shape[0]):
+        x, ok, chem = _transit_from(levels[j], u[j], i_chg[j], p_terminal_w, r_ohm, q_as, i_dis_a, soc_min)
+        after[j] = x if ok else np.nan
 
 
 @inlined

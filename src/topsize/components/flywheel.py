@@ -22,7 +22,8 @@ import sys
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from topsize.components.base import ComponentSpec, Production, Prepared, Size, inlined, pack, record_dtype, signals
+from topsize.components.base import (ComponentSpec, Production, Prepared, Size, compiled, inlined, pack, record_dtype,
+                                     signals)
 from topsize.components.scale import SizeBounds
 
 
@@ -104,8 +105,7 @@ def run(r, s, p_request_w):
     """Deliver ``p_request_w`` at the wheels through the CVT (negative: absorb), within what the rotor
     holds and can take, with its bearing drag (equations 3-34, 3-35): (state, flow)."""
     e = s.energy_j
-    w_f = np.sqrt(2.0 * max(e, 0.0) / r.inertia_kg_m2)
-    spin = r.loss_torque_nm * (0.5 + 0.5 * w_f / r.w_max_rad_s) * w_f
+    spin = _spin_loss_j(r, e)
     eta = r.cvt_efficiency
     if p_request_w > 0.0:
         p = min(p_request_w, max((e - r.e_min_j - spin) * eta, 0.0))
@@ -134,13 +134,46 @@ def transit(r, level, p_request_w):
     """Usable share after one step delivering ``p_request_w`` at the wheels: (share, deliverable, energy
     released)."""
     e = r.e_min_j + level * (r.e_max_j - r.e_min_j)
+    return _transit_from(r, e, _spin_loss_j(r, e), p_request_w)
+
+
+@inlined
+def _spin_loss_j(r, e):
+    """The bearing drag's energy over one step with ``e`` stored."""
     w_f = np.sqrt(2.0 * max(e, 0.0) / r.inertia_kg_m2)
-    spin = r.loss_torque_nm * (0.5 + 0.5 * w_f / r.w_max_rad_s) * w_f
+    return r.loss_torque_nm * (0.5 + 0.5 * w_f / r.w_max_rad_s) * w_f
+
+
+@inlined
+def _transit_from(r, e, spin, p_request_w):
+    """:func:`transit` from a stored energy ``e`` whose drag ``spin`` is known, without branches on the level (so
+    that a loop of it over a grid's levels vectorises)."""
     drawn = p_request_w / r.cvt_efficiency if p_request_w > 0.0 else p_request_w * r.cvt_efficiency
     e_new = min(e - spin - drawn, r.e_max_j)     # a full rotor takes no more (the brakes take the rest)
     # idle, it may coast below its lowest CVT speed; it cannot deliver from there
-    ok = abs(p_request_w) <= r.p_max_w * (1.0 + 1e-12) and (p_request_w <= 0.0 or e_new >= r.e_min_j)
+    ok = (abs(p_request_w) <= r.p_max_w * (1.0 + 1e-12)) & ((p_request_w <= 0.0) | (e_new >= r.e_min_j))
     return max((e_new - r.e_min_j) / (r.e_max_j - r.e_min_j), 0.0), ok, e - e_new
+
+
+@inlined
+def transit_grid(r, lo, step, n_levels):
+    """What :func:`transit` computes from the level alone, at every level ``lo + j step`` of an energy
+    management's grid: (stored energy, drag)."""
+    e, spin = np.empty(n_levels), np.empty(n_levels)
+    for j in range(n_levels):
+        e[j] = r.e_min_j + (lo + j * step) * (r.e_max_j - r.e_min_j)
+        spin[j] = _spin_loss_j(r, e[j])
+    return e, spin
+
+
+@compiled
+def transit_levels(r, grid, p_request_w, after):
+    """Into ``after``: :func:`transit`'s share from every level of ``grid`` at ``p_request_w``, NaN where it is
+    infeasible (the same bits as :func:`transit`, one vectorised loop)."""
+    e, spin = grid
+    for j in range(e.shape[0]):
+        x, ok, released = _transit_from(r, e[j], spin[j], p_request_w)
+        after[j] = x if ok else np.nan
 
 
 def prepare(size_kj: np.ndarray, ctx) -> Prepared:

@@ -26,6 +26,10 @@ _CHARGE = {
     "nominal": "(record, state) -> the state an optimal energy management tables its costs at",
     "level_bounds": "(record) -> (lowest, highest) charge level an optimal energy management may use",
     "transit": "(record, level, power) -> the charge level after one step at that power",
+    "transit_grid": "(record, lowest level, level step, levels) -> what transit computes from the level alone, per "
+                    "level of the grid",
+    "transit_levels": "(record, grid, power, out) -> transit's level after one step from every level of the grid "
+                      "(NaN where infeasible)",
 }
 
 PROTOCOLS: dict[str, dict[str, str]] = {

@@ -22,7 +22,8 @@ import sys
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from topsize.components.base import ComponentSpec, Production, Prepared, Size, inlined, pack, record_dtype, signals
+from topsize.components.base import (ComponentSpec, Production, Prepared, Size, compiled, inlined, pack, record_dtype,
+                                     signals)
 from topsize.components.battery import current_for_power, terminal_power_w
 from topsize.components.part_catalogue import module_counts
 from topsize.components.scale import SizeBounds
@@ -190,15 +191,49 @@ def level_bounds(r):
 @inlined
 def transit(r, level, p_terminal_w):
     """State of energy after one step at terminal power: (state of energy, within the limits, internal power)."""
-    v = np.sqrt(r.v_min**2 + level * (r.v_max**2 - r.v_min**2))
-    i = current_for_power(p_terminal_w, v, _effective_resistance(r))
-    i_chg = min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0))
-    if i < -i_chg:
-        i = -i_chg          # a charge beyond its limit is held at it, as the junction does
-    v_new = v - i / r.c_f
-    after = (v_new * v_new - r.v_min**2) / (r.v_max**2 - r.v_min**2)
-    ok = np.isfinite(i) and i <= r.i_max_a and v_new >= r.v_min
-    return after, ok, v * i - 0.5 * i * i / r.c_f
+    v = _voltage_at(r, level)
+    return _transit_from(v, min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0)), p_terminal_w, _effective_resistance(r),
+                         r.c_f, r.v_min, r.v_max, r.i_max_a)
+
+
+@inlined
+def _voltage_at(r, level):
+    """The voltage at which the pack holds the share ``level`` of its usable energy."""
+    return np.sqrt(r.v_min**2 + level * (r.v_max**2 - r.v_min**2))
+
+
+@inlined
+def _transit_from(v, i_chg, p_terminal_w, reff, c_f, v_min, v_max, i_max_a):
+    """:func:`transit` from a voltage ``v`` whose charge-current limit ``i_chg`` is known, without branches (so that
+    a loop of it over a grid's levels vectorises; ``i - i == 0`` is ``isfinite(i)``)."""
+    i = current_for_power(p_terminal_w, v, reff)
+    i = -i_chg if i < -i_chg else i          # a charge beyond its limit is held at it, as the junction does
+    v_new = v - i / c_f
+    after = (v_new * v_new - v_min**2) / (v_max**2 - v_min**2)
+    ok = (i - i == 0.0) & (i <= i_max_a) & (v_new >= v_min)
+    return after, ok, v * i - 0.5 * i * i / c_f
+
+
+@inlined
+def transit_grid(r, lo, step, n_levels):
+    """What :func:`transit` computes from the level alone, at every level ``lo + j step`` of an energy
+    management's grid: (voltage, charge-current limit)."""
+    v, i_chg = np.empty(n_levels), np.empty(n_levels)
+    for j in range(n_levels):
+        v[j] = _voltage_at(r, lo + j * step)
+        i_chg[j] = min(r.i_max_a, max((r.v_max - v[j]) * r.c_f, 0.0))
+    return v, i_chg
+
+
+@compiled
+def transit_levels(r, grid, p_terminal_w, after):
+    """Into ``after``: :func:`transit`'s state of energy from every level of ``grid`` at ``p_terminal_w``, NaN
+    where it is infeasible (the same bits as :func:`transit`, one vectorised loop)."""
+    v, i_chg = grid
+    reff, c_f, v_min, v_max, i_max_a = _effective_resistance(r), r.c_f, r.v_min, r.v_max, r.i_max_a
+    for j in range(v.shape[0]):
+        x, ok, internal = _transit_from(v[j], i_chg[j], p_terminal_w, reff, c_f, v_min, v_max, i_max_a)
+        after[j] = x if ok else np.nan
 
 
 def prepare(size_wh: np.ndarray, ctx) -> Prepared:

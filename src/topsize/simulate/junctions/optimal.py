@@ -75,9 +75,21 @@ PENALTY = 1e12
 @inlined
 def interpolate(values, lo, step, x):
     """Linear interpolation on the uniform grid ``lo + j step``; infinite outside it."""
+    return interpolate_at(values, (x - lo) / step)
+
+
+@compiled
+def positions(x, lo, step):
+    """``x`` in place as positions ``(x - lo) / step`` on the grid ``lo + j step`` (one vectorised loop)."""
+    for i in range(x.shape[0]):
+        x[i] = (x[i] - lo) / step
+
+
+@inlined
+def interpolate_at(values, p):
+    """Linear interpolation at position ``p`` (in grid steps) of ``values``; infinite outside the grid and at NaN."""
     n = values.shape[0]
-    p = (x - lo) / step
-    if p < -1e-9 or p > n - 1 + 1e-9:
+    if not (p >= -1e-9 and p <= n - 1 + 1e-9):
         return np.inf
     j = min(max(int(p), 0), n - 2)
     f = min(max(p - j, 0.0), 1.0)
@@ -108,18 +120,24 @@ def dp_values(r_state, cost, request, ok, target, lo, hi, values):
     for i in range(n_levels):
         x = lo + i * step
         values[n_steps, i] = 0.0 if x >= target - 1e-9 else PENALTY * (1.0 + (target - x) / (hi - lo))
+    grid = STATE_STORE.transit_grid(r_state, lo, step, n_levels)
+    after = np.empty(n_levels)
     for t in range(n_steps - 1, -1, -1):
-        for i in range(n_levels):
-            x = lo + i * step
-            best = 3.0 * PENALTY
-            for k in range(n_commands):
-                if ok[t, k]:
-                    after, good, chem = STATE_STORE.transit(r_state, x, request[t, k])
-                    if good:
-                        v = cost[t, k] + interpolate(values[t + 1], lo, step, after)
-                        if v < best:
-                            best = v
-            values[t, i] = best
+        # commands outside, charges inside: the storage's transit from every charge of the grid and their positions
+        # on it in vectorised loops (transit_levels, positions; NaN where infeasible), then the cost-to-go; each
+        # charge compares its commands in the same order as a loop over commands per charge would, so the values
+        # are the same to the bit
+        best, ahead = values[t], values[t + 1]
+        best[:] = 3.0 * PENALTY
+        for k in range(n_commands):
+            if ok[t, k]:
+                STATE_STORE.transit_levels(r_state, grid, request[t, k], after)
+                positions(after, lo, step)
+                c = cost[t, k]
+                for i in range(n_levels):
+                    v = c + interpolate_at(ahead, after[i])
+                    if v < best[i]:
+                        best[i] = v
 
 
 @inlined
