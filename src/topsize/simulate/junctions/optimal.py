@@ -6,7 +6,8 @@ state is the charge of one storage (the arrangement's ``steered`` role: a batter
 ultracapacitor's or a flywheel's usable energy share); every other physics of a step is independent of it
 given the command, so one *stage table* per design holds, for every step and command, the energy drawn
 from the primary store (fuel, hydrogen, or the battery behind a DC/DC) and the power asked of the state
-storage; the storage's own ``transit`` then gives the next charge from any charge.
+storage; the storage's own ``transit`` then gives the next charge from any charge (``transit_levels``: from
+every charge of the DP's grid in one vectorised loop).
 
 * Dynamic programming (Bellman; the deterministic DP of Sundström and Guzzella's generic DP function):
   cost-to-go ``J_t(x) = min_u [c_t(u) + J_t+1(x')]`` on a grid of charges, backwards from a terminal set
