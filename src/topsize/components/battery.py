@@ -363,6 +363,17 @@ def transit_levels(r, grid, p_terminal_w, after):
         after[j] = x if ok else np.nan
 
 
+@compiled
+def transit_powers(r, level, powers, after, chem):
+    """Into ``after`` and ``chem``: :func:`transit` from ``level`` at each of ``powers`` (its charge, NaN where
+    infeasible, and its chemical power; the same bits as :func:`transit`, one vectorised loop)."""
+    u, i_chg = open_circuit_voltage(level, r.ocv_v), charge_current_limit_a(r, level)
+    r_ohm, q_as, i_dis_a, soc_min = r.r_ohm, r.q_as, r.i_dis_a, r.soc_min
+    for k in range(powers.shape[0]):
+        x, ok, chem[k] = _transit_from(level, u, i_chg, powers[k], r_ohm, q_as, i_dis_a, soc_min)
+        after[k] = x if ok else np.nan
+
+
 @inlined
 def idle(r, s):
     """A step with no current."""

@@ -176,6 +176,17 @@ def transit_levels(r, grid, p_request_w, after):
         after[j] = x if ok else np.nan
 
 
+@compiled
+def transit_powers(r, level, powers, after, released):
+    """Into ``after`` and ``released``: :func:`transit` from ``level`` at each of ``powers`` (its share, NaN where
+    infeasible, and the energy released; the same bits as :func:`transit`, one loop)."""
+    e = r.e_min_j + level * (r.e_max_j - r.e_min_j)
+    spin = _spin_loss_j(r, e)
+    for k in range(powers.shape[0]):
+        x, ok, released[k] = _transit_from(r, e, spin, powers[k])
+        after[k] = x if ok else np.nan
+
+
 def prepare(size_kj: np.ndarray, ctx) -> Prepared:
     f = ctx.components.flywheel
     safe = np.where(size_kj > 0, size_kj, 1.0)

@@ -30,6 +30,8 @@ _CHARGE = {
                     "level of the grid",
     "transit_levels": "(record, grid, power, out) -> transit's level after one step from every level of the grid "
                       "(NaN where infeasible)",
+    "transit_powers": "(record, level, powers, out, chemical out) -> transit from one level at each of several powers "
+                      "(level NaN where infeasible)",
 }
 
 PROTOCOLS: dict[str, dict[str, str]] = {

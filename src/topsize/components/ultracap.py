@@ -236,6 +236,18 @@ def transit_levels(r, grid, p_terminal_w, after):
         after[j] = x if ok else np.nan
 
 
+@compiled
+def transit_powers(r, level, powers, after, internal):
+    """Into ``after`` and ``internal``: :func:`transit` from ``level`` at each of ``powers`` (its state of
+    energy, NaN where infeasible, and its internal power; the same bits as :func:`transit`, one vectorised loop)."""
+    v = _voltage_at(r, level)
+    i_chg = min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0))
+    reff, c_f, v_min, v_max, i_max_a = _effective_resistance(r), r.c_f, r.v_min, r.v_max, r.i_max_a
+    for k in range(powers.shape[0]):
+        x, ok, internal[k] = _transit_from(v, i_chg, powers[k], reff, c_f, v_min, v_max, i_max_a)
+        after[k] = x if ok else np.nan
+
+
 def prepare(size_wh: np.ndarray, ctx) -> Prepared:
     """Packs of whole cells nearest ``size_wh`` of usable energy."""
     u = ctx.components.ultracap

@@ -200,16 +200,16 @@ def ecms_end_level(r_state, level, factor, reference, lo, hi, cost, request, ok)
     """The charge at the end of the trip on the stage tables under ECMS with equivalence factor ``factor``
     (``-inf`` where no command is feasible at some step)."""
     half = 0.5 * (hi - lo)
+    after, chem = np.empty(cost.shape[1]), np.empty(cost.shape[1])
     for t in range(cost.shape[0]):
         weight = factor * (1.0 - ((level - reference[t]) / half) ** 3)
+        STATE_STORE.transit_powers(r_state, level, request[t], after, chem)
         best, after_best = np.inf, -np.inf
         for k in range(cost.shape[1]):
-            if ok[t, k]:
-                after, good, chem = STATE_STORE.transit(r_state, level, request[t, k])
-                if good:
-                    h = cost[t, k] + weight * chem
-                    if h < best:
-                        best, after_best = h, after
+            if ok[t, k] and after[k] == after[k]:
+                h = cost[t, k] + weight * chem[k]
+                if h < best:
+                    best, after_best = h, after[k]
         if not np.isfinite(best):
             return -np.inf
         level = after_best
