@@ -325,8 +325,14 @@ def transit(r, level, p_terminal_w):
 
     A charge beyond the charge limit is held at it (the junction brakes the rest by friction, or the source
     gives less); a discharge beyond the discharge limit, or below the SOC window, is infeasible."""
-    return _transit_from(level, open_circuit_voltage(level, r.ocv_v), charge_current_limit_a(r, level), p_terminal_w,
-                         r.r_ohm, r.q_as, r.i_dis_a, r.soc_min)
+    u, i_chg = _level_terms(r, level)
+    return _transit_from(level, u, i_chg, p_terminal_w, r.r_ohm, r.q_as, r.i_dis_a, r.soc_min)
+
+
+@inlined
+def _level_terms(r, level):
+    """What :func:`transit` computes from the level alone: (OCV, charge-current limit)."""
+    return open_circuit_voltage(level, r.ocv_v), charge_current_limit_a(r, level)
 
 
 @inlined
@@ -347,8 +353,7 @@ def transit_grid(r, lo, step, n_levels):
     levels, u, i_chg = np.empty(n_levels), np.empty(n_levels), np.empty(n_levels)
     for j in range(n_levels):
         levels[j] = lo + j * step
-        u[j] = open_circuit_voltage(levels[j], r.ocv_v)
-        i_chg[j] = charge_current_limit_a(r, levels[j])
+        u[j], i_chg[j] = _level_terms(r, levels[j])
     return levels, u, i_chg
 
 
@@ -367,7 +372,7 @@ def transit_levels(r, grid, p_terminal_w, after):
 def transit_powers(r, level, powers, after, chem):
     """Into ``after`` and ``chem``: :func:`transit` from ``level`` at each of ``powers`` (its charge, NaN where
     infeasible, and its chemical power; the same bits as :func:`transit`, one vectorised loop)."""
-    u, i_chg = open_circuit_voltage(level, r.ocv_v), charge_current_limit_a(r, level)
+    u, i_chg = _level_terms(r, level)
     r_ohm, q_as, i_dis_a, soc_min = r.r_ohm, r.q_as, r.i_dis_a, r.soc_min
     for k in range(powers.shape[0]):
         x, ok, chem[k] = _transit_from(level, u, i_chg, powers[k], r_ohm, q_as, i_dis_a, soc_min)

@@ -133,8 +133,15 @@ def level_bounds(r):
 def transit(r, level, p_request_w):
     """Usable share after one step delivering ``p_request_w`` at the wheels: (share, deliverable, energy
     released)."""
+    e, spin = _level_terms(r, level)
+    return _transit_from(r, e, spin, p_request_w)
+
+
+@inlined
+def _level_terms(r, level):
+    """What :func:`transit` computes from the level alone: (stored energy, drag over the step)."""
     e = r.e_min_j + level * (r.e_max_j - r.e_min_j)
-    return _transit_from(r, e, _spin_loss_j(r, e), p_request_w)
+    return e, _spin_loss_j(r, e)
 
 
 @inlined
@@ -161,8 +168,7 @@ def transit_grid(r, lo, step, n_levels):
     management's grid: (stored energy, drag)."""
     e, spin = np.empty(n_levels), np.empty(n_levels)
     for j in range(n_levels):
-        e[j] = r.e_min_j + (lo + j * step) * (r.e_max_j - r.e_min_j)
-        spin[j] = _spin_loss_j(r, e[j])
+        e[j], spin[j] = _level_terms(r, lo + j * step)
     return e, spin
 
 
@@ -180,8 +186,7 @@ def transit_levels(r, grid, p_request_w, after):
 def transit_powers(r, level, powers, after, released):
     """Into ``after`` and ``released``: :func:`transit` from ``level`` at each of ``powers`` (its share, NaN where
     infeasible, and the energy released; the same bits as :func:`transit`, one loop)."""
-    e = r.e_min_j + level * (r.e_max_j - r.e_min_j)
-    spin = _spin_loss_j(r, e)
+    e, spin = _level_terms(r, level)
     for k in range(powers.shape[0]):
         x, ok, released[k] = _transit_from(r, e, spin, powers[k])
         after[k] = x if ok else np.nan

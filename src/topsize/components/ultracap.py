@@ -146,7 +146,7 @@ def limits(r, s):
     """Terminal power at the current limits and at the edges of the voltage window (W)."""
     v = s.voltage_v
     i_dis = min(r.i_max_a, max((v - r.v_min) * r.c_f, 0.0))
-    i_chg = min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0))
+    i_chg = _charge_limit_a(r, v)
     reff = _effective_resistance(r)
     return terminal_power_w(-i_chg, v, reff), terminal_power_w(i_dis, v, reff)
 
@@ -155,7 +155,7 @@ def limits(r, s):
 def current_limits(r, s):
     """(-charge current limit, discharge current limit) in A, the voltage window included."""
     v = s.voltage_v
-    return -min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0)), min(r.i_max_a, max((v - r.v_min) * r.c_f, 0.0))
+    return -_charge_limit_a(r, v), min(r.i_max_a, max((v - r.v_min) * r.c_f, 0.0))
 
 
 @inlined
@@ -191,15 +191,22 @@ def level_bounds(r):
 @inlined
 def transit(r, level, p_terminal_w):
     """State of energy after one step at terminal power: (state of energy, within the limits, internal power)."""
-    v = _voltage_at(r, level)
-    return _transit_from(v, min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0)), p_terminal_w, _effective_resistance(r),
-                         r.c_f, r.v_min, r.v_max, r.i_max_a)
+    v, i_chg = _level_terms(r, level)
+    return _transit_from(v, i_chg, p_terminal_w, _effective_resistance(r), r.c_f, r.v_min, r.v_max, r.i_max_a)
 
 
 @inlined
-def _voltage_at(r, level):
-    """The voltage at which the pack holds the share ``level`` of its usable energy."""
-    return np.sqrt(r.v_min**2 + level * (r.v_max**2 - r.v_min**2))
+def _level_terms(r, level):
+    """What :func:`transit` computes from the level alone: the voltage at which the pack holds the share ``level``
+    of its usable energy, and the charge-current limit there."""
+    v = np.sqrt(r.v_min**2 + level * (r.v_max**2 - r.v_min**2))
+    return v, _charge_limit_a(r, v)
+
+
+@inlined
+def _charge_limit_a(r, v):
+    """The charge current the pack takes at voltage ``v`` (A): its limit, and no more than fills it."""
+    return min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0))
 
 
 @inlined
@@ -220,8 +227,7 @@ def transit_grid(r, lo, step, n_levels):
     management's grid: (voltage, charge-current limit)."""
     v, i_chg = np.empty(n_levels), np.empty(n_levels)
     for j in range(n_levels):
-        v[j] = _voltage_at(r, lo + j * step)
-        i_chg[j] = min(r.i_max_a, max((r.v_max - v[j]) * r.c_f, 0.0))
+        v[j], i_chg[j] = _level_terms(r, lo + j * step)
     return v, i_chg
 
 
@@ -240,8 +246,7 @@ def transit_levels(r, grid, p_terminal_w, after):
 def transit_powers(r, level, powers, after, internal):
     """Into ``after`` and ``internal``: :func:`transit` from ``level`` at each of ``powers`` (its state of
     energy, NaN where infeasible, and its internal power; the same bits as :func:`transit`, one vectorised loop)."""
-    v = _voltage_at(r, level)
-    i_chg = min(r.i_max_a, max((r.v_max - v) * r.c_f, 0.0))
+    v, i_chg = _level_terms(r, level)
     reff, c_f, v_min, v_max, i_max_a = _effective_resistance(r), r.c_f, r.v_min, r.v_max, r.i_max_a
     for k in range(powers.shape[0]):
         x, ok, internal[k] = _transit_from(v, i_chg, powers[k], reff, c_f, v_min, v_max, i_max_a)
