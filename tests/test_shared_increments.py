@@ -47,6 +47,12 @@ def test_shorter_increments_read_from_a_longer_run_equal_their_own_simulation():
         evaluation, metrics = shared.evaluate_with_metrics(genes)
         expected_evaluation, expected = alone.evaluate_with_metrics(genes)
         pd.testing.assert_frame_equal(metrics, expected)
+        # the counts: what the shorter increment read it did not simulate, and read plus simulated is what it
+        # simulates alone, designs and design-steps (topsize.sizing.counts)
+        assert shared.counts.shared == found and shared.counts.simulated == 0
+        assert shared.counts.shared_steps == alone.counts.simulated_steps > 0
+        assert shared.counts.simulated + shared.counts.shared == alone.counts.simulated
+        assert shared.counts.ruled_out == alone.counts.ruled_out == np.sum(at_four["reason"].str.startswith("mass"))
         np.testing.assert_array_equal(evaluation.objectives, expected_evaluation.objectives)
         np.testing.assert_array_equal(evaluation.violation, expected_evaluation.violation)
         if repeat == 1:

@@ -17,7 +17,7 @@ from topsize.errors import TopsizeError
 from topsize.objectives import parse_objective
 from topsize.optimise import make_settings
 from topsize.sizing.run import build_problem, vehicle_of
-from topsize.simulate import cycle_steps
+from topsize.simulate import cycle_steps, resolve_cycle
 from topsize.studies import Increments, list_studies, load_study, run_study
 from topsize.studies.cases import expand
 from topsize.topologies import load_topology
@@ -194,6 +194,25 @@ def test_two_workers_and_a_rerun_give_the_same_tables(cli_run, study_file, tmp_p
     assert_same_tables({k: v for k, v in parallel.tables.items() if k in reference},
                        {k: v for k, v in serial.tables.items() if k in reference})
     assert parallel.summary["workers"] == 2 and parallel.summary["cases"] == 6
+    # the simulation counts: every evaluated design was ruled out, read from a longer increment or simulated;
+    # in one process a chain is one task, so its shorter increment reads designs from the longer one, while
+    # two workers cut the chains into one-case tasks; the same tables mean the same designs evaluated, so what
+    # both runs cost without the sharing (simulated + read) is the same
+    samples = resolve_cycle("nedc").n_samples           # a case of increment k runs k samples - 1 steps
+    for run in (parallel, serial):
+        counts = run.summary["simulations"]
+        for case in counts["cases"]:
+            assert case["evaluations"] == case["ruled_out"] + case["shared"] + case["simulated"] > 0
+            assert 0 < case["simulated_steps"] <= case["simulated"] * (case["increment"] * samples - 1)
+            assert case["shared_steps"] <= case["shared"] * (case["increment"] * samples - 1)
+        for key, value in counts["total"].items():
+            assert value == sum(case[key] for case in counts["cases"])
+    cost = {name: {(c["case"]): (c["simulated"] + c["shared"], c["simulated_steps"] + c["shared_steps"])
+                   for c in run.summary["simulations"]["cases"]} for name, run in (("parallel", parallel), ("serial", serial))}
+    assert cost["parallel"] == cost["serial"]
+    assert parallel.summary["simulations"]["total"]["shared"] == 0 < serial.summary["simulations"]["total"]["shared"]
+    shorter = [c for c in serial.summary["simulations"]["cases"] if c["increment"] == 1]
+    assert all(c["shared"] > 0 and c["shared_steps"] > 0 for c in shorter)
 
 
 @pytest.mark.slow

@@ -199,3 +199,26 @@ def _bench_study(spec: str, quick: bool, workers: list[int] | None, scheduler: s
         table.add_row(f"{r['workers']} ({r['executed_on']})", f"{r['seconds']:.1f}", f"{r['cpu_seconds']:.1f}",
                       f"{r['designs']:,}", f"{r['design_seconds_per_second']:.3g}", f"{first / r['seconds']:.2f}")
     output_console().print(table)
+    for r in results:
+        output_console().print(simulations_table(r))
+
+
+def simulations_table(result: dict) -> Table:
+    """A study run's simulations per case (:mod:`topsize.sizing.counts`): what each case's optimiser evaluated,
+    ruled out, read from a longer increment and simulated, and the design-seconds simulated with and without
+    that sharing."""
+    where = f"{result['workers']} worker{'s' if result['workers'] != 1 else ''}"
+    table = Table(title=f"simulations per case, {where} (design-seconds: the kernel's steps, without sharing = "
+                        "simulated + read)")
+    for column in ("case", "evaluated", "ruled out", "read from longer", "simulated", "design-s simulated",
+                   "design-s without sharing", "saved"):
+        table.add_column(column, justify="right")
+    rows = result["simulations"]["cases"]
+    for row in [*rows, {"case": None, "evaluations": sum(r["evaluations"] for r in rows),
+                        **result["simulations"]["total"]}]:
+        label = "all" if row["case"] is None else f"{row['case']} {row['scenario']} / {row['cycle']} x{row['increment']}"
+        simulated, without = row["simulated_steps"], row["simulated_steps"] + row["shared_steps"]
+        table.add_row(label, f"{row['evaluations']:,}", f"{row['ruled_out']:,}", f"{row['shared']:,}",
+                      f"{row['simulated']:,}", f"{simulated:.3g}", f"{without:.3g}",
+                      f"{1 - simulated / without:.1%}" if without else "-")
+    return table

@@ -8,7 +8,11 @@ tables; no report), once per worker count (default: 1, then every usable core). 
 * design-seconds per second: every evaluated design times the seconds of its case's cycle
   (repeated), over the wall time. This is the work the study stands for; what the run does not
   simulate (designs outside the mass window, designs a longer increment already simulated, the rest
-  of a cycle after a failure) makes the figure higher, as it should for a measure of the study's speed.
+  of a cycle after a failure) makes the figure higher, as it should for a measure of the study's speed;
+* the simulations, per case and in all (:mod:`topsize.sizing.counts`): designs ruled out before their cycle,
+  read from a longer increment's snapshots, and simulated, with the design-seconds simulated and the
+  design-seconds the same run simulates without the sharing (simulated plus read: the metrics, and so the
+  optimiser's path, are the same either way).
 """
 
 from __future__ import annotations
@@ -42,4 +46,5 @@ def measure_study(spec: str, quick: bool, workers: int | None = None, scheduler:
         "cpu_seconds": client_cpu + (summary["task_cpu_seconds"] if on_workers else 0.0),
         "designs": int(summary["evaluations"]),
         "design_seconds_per_second": summary["design_seconds"] / wall,
+        "simulations": summary["simulations"],
     }

@@ -14,6 +14,8 @@ design that misses a performance limit is ruled out before the cycle too (its fi
 :class:`JournalledProblem` adds resume: it answers batches a journal holds and journals the rest; it
 describes the designs the journal holds from their journalled metrics, without simulating them again.
 ``splitter`` (:class:`topsize.execution.batches.SplitBatches`) spreads a large batch over workers.
+``counts`` (:class:`topsize.sizing.counts.SimulationCount`) says how many designs this process ruled out,
+simulated and read from a longer increment.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ from topsize.performance.settings import PerformanceSettings
 from topsize.simulate.evaluate import Evaluator
 from topsize.simulate.metrics import metric_columns, metrics_table, static_columns
 from topsize.simulate.road import CycleSteps
+from topsize.sizing.counts import SimulationCount
 from topsize.sizing.design import Design
 from topsize.store.journal import CaseJournal, gene_key
 from topsize.topologies import PLACEHOLDERS, Topology
@@ -68,6 +71,7 @@ class PowertrainProblem:
         self.splitter = None   # e.g. topsize.execution.batches.SplitBatches: large batches on many workers
         # (IncrementShare, this problem's repeats): a study chain's shorter increments read from longer ones
         self.share = None
+        self.counts = SimulationCount()
         self.n_obj = len(objectives)
         # the life-cycle columns are built for a batch only when an objective ranks by one or the metrics are kept
         self._ranks_by_lifecycle = any(o.metric in lifecycle_units(MASS_PARTS) for o in self.objectives)
@@ -144,8 +148,9 @@ class PowertrainProblem:
     def _cycle_metrics(self, batch, rows: list[dict | None]) -> pd.DataFrame:
         """The batch's cycle metrics in its order: its designs without a journal row simulated, the others read."""
         missing = np.array([i for i, row in enumerate(rows) if row is None], dtype=np.int64)
-        simulated = metrics_table(self.evaluator.run(batch if missing.size == batch.n else batch.take(missing)),
-                                  self.steps.distance_m, self.components)
+        run = self.evaluator.run(batch if missing.size == batch.n else batch.take(missing))
+        self.counts.add_simulated(run.status)
+        simulated = metrics_table(run, self.steps.distance_m, self.components)
         if missing.size == batch.n:
             return simulated
         read = pd.DataFrame([row for row in rows if row is not None])[list(simulated.columns)]
@@ -220,6 +225,7 @@ class PowertrainProblem:
             v = violation[batch.rows]
             run = np.flatnonzero(v == 0)
             skipped = np.flatnonzero(v > 0)
+            self.counts.add_ruled_out(skipped.size)
             if keep_metrics and skipped.size:
                 part = batch.take(skipped)
                 parts.append((part.rows, _with(static_columns(part), figures, skipped)))
@@ -240,12 +246,15 @@ class PowertrainProblem:
         (:mod:`topsize.sizing.shared_increments`), read from a longer increment's snapshots where it holds them;
         the designs simulated here are marked for the shorter increments to come."""
         if self.share is None or self.evaluator.management(part.topology) != "rule":
-            return metric_columns(self.evaluator.run(part), self.steps.distance_m, self.components, lifecycle=lifecycle)
+            run = self.evaluator.run(part)
+            self.counts.add_simulated(run.status)
+            return metric_columns(run, self.steps.distance_m, self.components, lifecycle=lifecycle)
         share, repeat = self.share
         pieces, found = [], np.zeros(part.n, dtype=bool)
         shared = share.found(repeat, genes)
         if shared is not None:
             positions, run = shared
+            self.counts.add_shared(run.status)
             pieces.append((positions, metric_columns(run, self.steps.distance_m, self.components, lifecycle=lifecycle)))
             found[positions] = True
         missing = np.flatnonzero(~found)
@@ -253,6 +262,7 @@ class PowertrainProblem:
             simulated = part if missing.size == part.n else part.take(missing)
             shorter, marks = share.marks(repeat)
             run = self.evaluator.run(simulated, marks=marks if shorter else None)
+            self.counts.add_simulated(run.status)
             if shorter:
                 share.keep(genes[missing], run, shorter, marks)
             pieces.append((missing, metric_columns(run, self.steps.distance_m, self.components, lifecycle=lifecycle)))

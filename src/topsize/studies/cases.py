@@ -174,12 +174,13 @@ def optimise_case(case: Case, journal: RelayedJournal | None = None, start: np.n
 
 
 def _case_result(case: Case, outcome) -> dict:
-    """Table rows of a case; run time is kept apart so that a resumed run's tables equal a fresh one's."""
+    """Table rows of a case; run time and the simulation counts (:mod:`topsize.sizing.counts`: a resumed case
+    reads what its journal holds instead) are kept apart so that a resumed run's tables equal a fresh one's."""
     key = {"scenario": case.scenario, "cycle": case.cycle, "increment": case.increment,
            "range_km": outcome.problem.steps.distance_m / 1e3}
     evaluations = int(outcome.result.evaluations)
     common = {"case": case.index, "evaluations": evaluations, "seconds": float(outcome.result.seconds),
-              "history": _history(case, outcome)}
+              "simulations": outcome.problem.counts.as_dict(), "history": _history(case, outcome)}
     checks = {"warnings": "; ".join(outcome.warnings())}
     spread = seed_spread(outcome)
     if spread is not None:

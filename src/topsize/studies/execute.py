@@ -215,11 +215,18 @@ def run_cases(cases: list[Case], out: Path | None, workers: int | None, schedule
                         journals[index].finish(result, designs)
                     results[index] = result
                     client.case_done(index)
-                    log(f"case {index} ({result_label(result)}) done: {result['evaluations']} designs in "
-                        f"{result['seconds']:.1f} s on {done.worker}")
+                    log(f"case {index} ({result_label(result)}) done: {result['evaluations']} designs "
+                        f"({simulated_label(result)}) in {result['seconds']:.1f} s on {done.worker}")
         where = executor.where
         count = executor.workers
     return CasesRun([results[c.index] for c in cases], count, where)
+
+
+def simulated_label(result: dict) -> str:
+    """What a case simulated (:mod:`topsize.sizing.counts`), for the run log."""
+    counts = result.get("simulations", {})
+    return (f"{counts.get('simulated', 0)} simulated, {counts.get('shared', 0)} read from a longer increment, "
+            f"{counts.get('ruled_out', 0)} ruled out")
 
 
 def result_label(result: dict) -> str:

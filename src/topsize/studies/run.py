@@ -38,6 +38,7 @@ import pandas as pd
 from topsize.config import resolved
 from topsize.execution import plan_workers
 from topsize.simulate import resolve_cycle
+from topsize.sizing.counts import total
 from topsize.store.atomic import read_table, write_atomic, write_json, write_table
 from topsize.store.run_folder import open_run_folder, prepare_run_folder, run_finished
 from topsize.studies.cases import expand, scenario_configs, tables
@@ -90,6 +91,7 @@ def _run(study: StudyConfig, cases: list, out: Path | None, workers: int | None,
         "seconds": time.perf_counter() - started,
         "evaluations": int(sum(r.get("evaluations", 0) for r in results)),
         "design_seconds": design_seconds(cases, results),
+        "simulations": simulations(cases, results),
         "task_cpu_seconds": float(sum(r.get("cpu_seconds", 0.0) for r in results)),
         "tables": sorted(frames),
         "complete": True,
@@ -110,6 +112,17 @@ def design_seconds(cases: list, results: list[dict]) -> float:
     simulation work the study stands for (``topsize bench --study`` divides it by the wall time)."""
     samples = {c.cycle: resolve_cycle(c.config["cycle"]).n_samples for c in cases}
     return float(sum(r.get("evaluations", 0) * (c.increment * samples[c.cycle] - 1) for c, r in zip(cases, results)))
+
+
+def simulations(cases: list, results: list[dict]) -> dict:
+    """The study's simulation counts (:mod:`topsize.sizing.counts`): their ``total`` over the cases, and each
+    case's (``cases``: its index, scenario, cycle and increment, the designs its optimiser evaluated, its
+    counts). A case finished by an earlier run (resume) counts what that run counted (zeros for a run of an
+    older topsize, which did not count)."""
+    rows = [{"case": c.index, "scenario": c.scenario, "cycle": c.cycle, "increment": c.increment,
+             "evaluations": int(r.get("evaluations", 0)), **total([r.get("simulations", {})])}
+            for c, r in zip(cases, results)]
+    return {"total": total([r.get("simulations", {}) for r in results]), "cases": rows}
 
 
 def _note(out: Path | None, message: str) -> None:
