@@ -207,7 +207,7 @@ def test_two_workers_and_a_rerun_give_the_same_tables(cli_run, study_file, tmp_p
             assert case["shared_steps"] <= case["shared"] * (case["increment"] * samples - 1)
         for key, value in counts["total"].items():
             assert value == sum(case[key] for case in counts["cases"])
-    cost = {name: {(c["case"]): (c["simulated"] + c["shared"], c["simulated_steps"] + c["shared_steps"])
+    cost = {name: {c["case"]: (c["simulated"] + c["shared"], c["simulated_steps"] + c["shared_steps"])
                    for c in run.summary["simulations"]["cases"]} for name, run in (("parallel", parallel), ("serial", serial))}
     assert cost["parallel"] == cost["serial"]
     assert parallel.summary["simulations"]["total"]["shared"] == 0 < serial.summary["simulations"]["total"]["shared"]

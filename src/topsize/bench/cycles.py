@@ -217,8 +217,8 @@ def simulations_table(result: dict) -> Table:
     for row in [*rows, {"case": None, "evaluations": sum(r["evaluations"] for r in rows),
                         **result["simulations"]["total"]}]:
         label = "all" if row["case"] is None else f"{row['case']} {row['scenario']} / {row['cycle']} x{row['increment']}"
-        simulated, without = row["simulated_steps"], row["simulated_steps"] + row["shared_steps"]
+        without = row["simulated_steps"] + row["shared_steps"]
         table.add_row(label, f"{row['evaluations']:,}", f"{row['ruled_out']:,}", f"{row['shared']:,}",
-                      f"{row['simulated']:,}", f"{simulated:.3g}", f"{without:.3g}",
-                      f"{1 - simulated / without:.1%}" if without else "-")
+                      f"{row['simulated']:,}", f"{row['simulated_steps']:.3g}", f"{without:.3g}",
+                      f"{row['shared_steps'] / without:.1%}" if without else "-")
     return table

@@ -148,8 +148,7 @@ class PowertrainProblem:
     def _cycle_metrics(self, batch, rows: list[dict | None]) -> pd.DataFrame:
         """The batch's cycle metrics in its order: its designs without a journal row simulated, the others read."""
         missing = np.array([i for i, row in enumerate(rows) if row is None], dtype=np.int64)
-        run = self.evaluator.run(batch if missing.size == batch.n else batch.take(missing))
-        self.counts.add_simulated(run.status)
+        run = self._simulate(batch if missing.size == batch.n else batch.take(missing))
         simulated = metrics_table(run, self.steps.distance_m, self.components)
         if missing.size == batch.n:
             return simulated
@@ -246,9 +245,7 @@ class PowertrainProblem:
         (:mod:`topsize.sizing.shared_increments`), read from a longer increment's snapshots where it holds them;
         the designs simulated here are marked for the shorter increments to come."""
         if self.share is None or self.evaluator.management(part.topology) != "rule":
-            run = self.evaluator.run(part)
-            self.counts.add_simulated(run.status)
-            return metric_columns(run, self.steps.distance_m, self.components, lifecycle=lifecycle)
+            return metric_columns(self._simulate(part), self.steps.distance_m, self.components, lifecycle=lifecycle)
         share, repeat = self.share
         pieces, found = [], np.zeros(part.n, dtype=bool)
         shared = share.found(repeat, genes)
@@ -261,14 +258,19 @@ class PowertrainProblem:
         if missing.size:
             simulated = part if missing.size == part.n else part.take(missing)
             shorter, marks = share.marks(repeat)
-            run = self.evaluator.run(simulated, marks=marks if shorter else None)
-            self.counts.add_simulated(run.status)
+            run = self._simulate(simulated, marks=marks if shorter else None)
             if shorter:
                 share.keep(genes[missing], run, shorter, marks)
             pieces.append((missing, metric_columns(run, self.steps.distance_m, self.components, lifecycle=lifecycle)))
         if len(pieces) == 1 and pieces[0][0].size == part.n and (pieces[0][0] == np.arange(part.n)).all():
             return pieces[0][1]
         return stacked(pieces, part.n)
+
+    def _simulate(self, batch, marks: np.ndarray | None = None):
+        """The cycle kernel's run of the batch (:meth:`topsize.simulate.Evaluator.run`), counted."""
+        run = self.evaluator.run(batch, marks=marks)
+        self.counts.add_simulated(run.status)
+        return run
 
     def _performance(self, batch, static_v: np.ndarray, violation: np.ndarray, reason: np.ndarray) -> pd.DataFrame | None:
         """The performance figures of the batch's designs that meet the static limits (NaN for the others),
