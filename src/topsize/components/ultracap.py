@@ -144,11 +144,9 @@ def _effective_resistance(r):
 @inlined
 def limits(r, s):
     """Terminal power at the current limits and at the edges of the voltage window (W)."""
-    v = s.voltage_v
-    i_dis = min(r.i_max_a, max((v - r.v_min) * r.c_f, 0.0))
-    i_chg = _charge_limit_a(r, v)
+    i_lo, i_hi = current_limits(r, s)
     reff = _effective_resistance(r)
-    return terminal_power_w(-i_chg, v, reff), terminal_power_w(i_dis, v, reff)
+    return terminal_power_w(i_lo, s.voltage_v, reff), terminal_power_w(i_hi, s.voltage_v, reff)
 
 
 @inlined
